@@ -1,0 +1,25 @@
+# The world: scene loading, Embree geometry, SDF, navmesh (no LibTorch, no GL here).
+file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(ENGINE_SOURCES)
+  add_library(engine STATIC ${ENGINE_SOURCES})
+else()
+  add_library(engine INTERFACE)
+endif()
+get_target_property(_engine_type engine TYPE)
+if(_engine_type STREQUAL "INTERFACE_LIBRARY")
+  target_include_directories(engine INTERFACE ${CMAKE_SOURCE_DIR})
+else()
+  find_package(Threads REQUIRED)
+  find_package(tinyobjloader REQUIRED)
+  # Debian's librecast-dev ships headers and shared libraries but no CMake config.
+  find_path(RECAST_INCLUDE_DIR Recast.h PATH_SUFFIXES recastnavigation REQUIRED)
+  find_library(RECAST_LIBRARY Recast REQUIRED)
+  find_library(DETOUR_LIBRARY Detour REQUIRED)
+  target_include_directories(engine PUBLIC ${CMAKE_SOURCE_DIR})
+  target_include_directories(engine SYSTEM PRIVATE ${RECAST_INCLUDE_DIR})
+  target_link_libraries(engine PUBLIC embree tinygltf nlohmann_json::nlohmann_json
+    PRIVATE tinyobjloader::tinyobjloader ${DETOUR_LIBRARY} ${RECAST_LIBRARY} Threads::Threads)
+  # Where the shipped assets live by default; DIP_ASSETS overrides it at run time.
+  target_compile_definitions(engine PRIVATE DIP_DEFAULT_ASSET_DIR="${DIP_ASSET_DIR}")
+  dip_set_warnings(engine)
+endif()
