@@ -8,6 +8,15 @@
 
 namespace dip {
 
+at::Tensor SkeletonRestJoints(at::ScalarType dtype) {
+  auto t = torch::zeros({kNumJoints, 3}, torch::kDouble);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto p = RestPosition(j);
+    for (int a = 0; a < 3; ++a) t[j][a] = p[a];
+  }
+  return t.to(dtype);
+}
+
 at::Tensor PoseToLocalRotations(const at::Tensor& pose) {
   auto lead = pose.sizes().vec();
   lead.pop_back();

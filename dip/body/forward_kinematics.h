@@ -10,6 +10,9 @@ struct Kinematics {
   at::Tensor joints;     // [..., 22, 3] world
 };
 
+// The skeleton's rest joints (dip/body/skeleton.h) as a [22, 3] tensor.
+at::Tensor SkeletonRestJoints(at::ScalarType dtype = at::kFloat);
+
 // pose [..., 69]; rest_joints [22, 3] body-frame rest positions (pelvis at the origin).
 Kinematics ForwardKinematics(const at::Tensor& pose, const at::Tensor& rest_joints);
 
