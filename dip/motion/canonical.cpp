@@ -26,7 +26,8 @@ at::Tensor Transform(const at::Tensor& pose, double yaw, const at::Tensor& t_bef
 
 }  // namespace
 
-Placement BodyPlacement(const at::Tensor& pose, int64_t frame, const at::Tensor& rest_joints) {
+Placement BodyPlacement(const at::Tensor& pose, int64_t frame, const at::Tensor& rest_joints,
+                        double floor_height) {
   auto p = pose.select(0, frame).to(at::kDouble);
   auto k = ForwardKinematics(p, rest_joints.to(at::kDouble));
   auto right = (k.joints[kRightHip] - k.joints[kLeftHip]);
@@ -35,7 +36,8 @@ Placement BodyPlacement(const at::Tensor& pose, int64_t frame, const at::Tensor&
   const double fx = -ry, fy = rx;
   Placement pl;
   pl.yaw = std::atan2(-fx, fy);
-  for (int a = 0; a < 3; ++a) pl.translation[a] = k.joints[kPelvis][a].item<double>();
+  for (int a = 0; a < 2; ++a) pl.translation[a] = k.joints[kPelvis][a].item<double>();
+  pl.translation[2] = floor_height;
   return pl;
 }
 

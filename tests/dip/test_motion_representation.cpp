@@ -50,12 +50,13 @@ TEST_CASE("features: pose <-> 135-d features round trip") {
   CHECK(MaxAbs(norm.Denormalize(norm.Normalize(f.to(torch::kFloat))) - f.to(torch::kFloat)) < 1e-5);
 }
 
-TEST_CASE("canonical: first frame at the origin facing +y, exact inverse") {
+TEST_CASE("canonical: first frame above the origin facing +y, height kept, exact inverse") {
   auto pose = RandomMotion(30, 2);
   auto rest = Rest();
   auto c = Canonicalize(pose, rest);
   auto k = ForwardKinematics(c.pose, rest);
-  CHECK(MaxAbs(k.joints[0][kPelvis]) < 1e-10);
+  CHECK(MaxAbs(k.joints[0][kPelvis].narrow(0, 0, 2)) < 1e-10);
+  CHECK(k.joints[0][kPelvis][2].item<double>() == doctest::Approx(pose[0][kTransOffset + 2].item<double>()));
   auto right = k.joints[0][kRightHip] - k.joints[0][kLeftHip];
   CHECK(std::abs(right[1].item<double>()) < 1e-10);  // hips along x
   CHECK(right[0].item<double>() > 0);                 // left hip at -x: facing +y
