@@ -1,5 +1,6 @@
 // ASF/AMC reader: CMU and HDM05 skeletons, units, the Acclaim rotation convention,
 // quirks (CRLF, Latin-1, unwrapped angles, missing bones) and error messages.
+#include "tests/temp_files.h"
 #include <doctest/doctest.h>
 #include <unistd.h>
 
@@ -25,19 +26,7 @@ const std::string kDir = std::string(DIP_TEST_DATA) + "/mocap/";
 constexpr double kUnit = 0.0254 / 0.45;  // metres per ASF length unit (length 0.45)
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-// Temporary files of this process, removed at exit.
-struct TempFiles {
-  std::vector<std::string> paths;
-  ~TempFiles() {
-    std::error_code ignored;
-    for (const std::string& p : paths) std::filesystem::remove(p, ignored);
-  }
-};
-std::string Remember(const std::string& path) {
-  static TempFiles files;
-  files.paths.push_back(path);
-  return path;
-}
+using dip_test::Remember;
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() /

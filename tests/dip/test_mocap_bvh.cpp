@@ -1,5 +1,6 @@
 // BVH reader and writer: channel orders, End Sites, units, cgspeed quirks, the round trip
 // write -> read, and error messages.
+#include "tests/temp_files.h"
 #include <doctest/doctest.h>
 #include <unistd.h>
 
@@ -25,19 +26,7 @@ namespace {
 const std::string kDir = std::string(DIP_TEST_DATA) + "/mocap/";
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-// Temporary files of this process, removed at exit.
-struct TempFiles {
-  std::vector<std::string> paths;
-  ~TempFiles() {
-    std::error_code ignored;
-    for (const std::string& p : paths) std::filesystem::remove(p, ignored);
-  }
-};
-std::string Remember(const std::string& path) {
-  static TempFiles files;
-  files.paths.push_back(path);
-  return path;
-}
+using dip_test::Remember;
 
 std::filesystem::path TempPath(const std::string& name) {
   const auto path = std::filesystem::temp_directory_path() /

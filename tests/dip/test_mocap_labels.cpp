@@ -1,4 +1,5 @@
 // Label table reader: columns by header name, types, paths, and error messages.
+#include "tests/temp_files.h"
 #include <doctest/doctest.h>
 #include <unistd.h>
 
@@ -19,19 +20,7 @@ namespace {
 
 const std::string kDir = std::string(DIP_TEST_DATA) + "/mocap/";
 
-// Temporary files of this process, removed at exit.
-struct TempFiles {
-  std::vector<std::string> paths;
-  ~TempFiles() {
-    std::error_code ignored;
-    for (const std::string& p : paths) std::filesystem::remove(p, ignored);
-  }
-};
-std::string Remember(const std::string& path) {
-  static TempFiles files;
-  files.paths.push_back(path);
-  return path;
-}
+using dip_test::Remember;
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() /
