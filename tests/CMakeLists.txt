@@ -17,7 +17,7 @@ function(dip_add_suite name folder)
   doctest_discover_tests(${name} ADD_LABELS 1)
 endfunction()
 
-dip_add_suite(dip_tests dip dip)
+dip_add_suite(dip_tests dip dip engine)  # engine: the goal-pose tests run on real scenes
 file(GLOB _engine_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*.cpp)
 if(_engine_tests)
   dip_add_suite(engine_tests engine engine)

@@ -7,11 +7,14 @@
 #include <string>
 
 #include "app/cli/command_registry.h"
+#include "dip/data/motion_dataset.h"
+#include "dip/planning/goal_pose.h"
 #include "engine/geometry/scene_geometry.h"
 #include "engine/interaction/goal_proposal.h"
 #include "engine/navigation/navmesh.h"
 #include "engine/scene/assets.h"
 #include "engine/scene/scene_loader.h"
+#include "engine/scene/scene_sdf_query.h"
 
 namespace dipcli {
 namespace {
@@ -21,7 +24,37 @@ struct SceneInfoArgs {
   std::string up = "auto";
   float scale = 1.0f;
   bool no_goals = false;
+  bool no_poses = false;
 };
+
+// The engine's interaction goal as the numbers dip's goal pose needs.
+dip::GoalPoseRequest ToGoalPoseRequest(const engine::InteractionGoal& g) {
+  dip::GoalPoseRequest r;
+  r.action = g.action == engine::InteractionAction::kSit ? dip::GoalAction::kSit : dip::GoalAction::kLie;
+  r.surface_height = g.surface_height;
+  const engine::Vec3* vecs[] = {&g.facing, &g.head_direction, &g.pelvis};
+  float* outs[] = {r.facing, r.head_direction, r.pelvis};
+  for (int i = 0; i < 3; ++i) {
+    outs[i][0] = vecs[i]->x;
+    outs[i][1] = vecs[i]->y;
+    outs[i][2] = vecs[i]->z;
+  }
+  return r;
+}
+
+// Fills goal->pose from the dataset's library and prints the result on one line.
+void AttachGoalPose(engine::InteractionGoal* goal, const dip::SceneQuery& query, const dip::GoalPoseLibrary& library) {
+  const dip::GoalPose p = dip::ProposeGoalPose(ToGoalPoseRequest(*goal), query, library);
+  if (!p.ok) {
+    std::printf("      goal pose: none: %s\n", p.message.c_str());
+    return;
+  }
+  goal->pose = p.pose;
+  std::printf("      goal pose: %s frame %d, pelvis %.3f m above the surface (%.3f m off target), penetration %.1f mm, "
+              "contact %.1f mm, %d steps, %.0f ms\n",
+              p.trial.c_str(), p.frame, p.pelvis_height, p.pelvis_offset, p.penetration * 1000.0f,
+              p.contact_distance * 1000.0f, p.iterations, p.milliseconds);
+}
 
 void PrintNavmesh(const char* label, const engine::Scene& scene, float radius) {
   engine::NavmeshOptions opt;
@@ -60,13 +93,25 @@ int Run(const SceneInfoArgs& a) {
   PrintNavmesh("planning", s, 0.2f);
   PrintNavmesh("evaluation", s, 0.05f);
   if (a.no_goals) return 0;
-  const engine::SceneGeometry g(s);
+  // The baked SDF (cached) for the goal poses, and the pose library from the dataset.
+  engine::SceneRuntime rt = engine::BuildSceneRuntime(s, engine::SceneRuntimeOptions{}, engine::CacheDir());
+  const engine::SceneGeometry& g = *rt.geometry;
+  std::shared_ptr<const dip::GoalPoseLibrary> library;
+  if (!a.no_poses) {
+    try {
+      library = dip::GoalPoseLibrary::Default();
+      std::printf("\ngoal pose library: %zu sit and %zu lie poses from %s\n", library->Count(dip::GoalAction::kSit),
+                  library->Count(dip::GoalAction::kLie), dip::DefaultDatasetDir().c_str());
+    } catch (const std::exception& e) {
+      std::printf("\ngoal poses: none: %s\n", e.what());
+    }
+  }
   std::printf("\ngoal proposals (surface height above the floor; pelvis and facing in world coordinates)\n");
   for (size_t i = 0; i < s.objects.size(); ++i) {
     const auto cat = s.objects[i].category;
     for (auto action : {engine::InteractionAction::kSit, engine::InteractionAction::kLie}) {
       if (action == engine::InteractionAction::kSit ? !engine::IsSittable(cat) : !engine::IsLieable(cat)) continue;
-      const auto goal = engine::ProposeGoal(s, g, static_cast<int>(i), action);
+      auto goal = engine::ProposeGoal(s, g, static_cast<int>(i), action);
       if (!goal.ok) {
         std::printf("  %-20s %-3s  none: %s\n", s.objects[i].name.c_str(), engine::ActionName(action), goal.message.c_str());
         continue;
@@ -81,6 +126,7 @@ int Run(const SceneInfoArgs& a) {
       if (action == engine::InteractionAction::kLie)
         std::printf(", head (%.2f, %.2f), %.2f m long", goal.head_direction.x, goal.head_direction.y, goal.lying_length);
       std::printf("; stand at (%.2f, %.2f)\n", goal.approach.x, goal.approach.y);
+      if (library) AttachGoalPose(&goal, *rt.query, *library);
     }
   }
   return 0;
@@ -94,6 +140,7 @@ const CommandRegistrar kSceneInfo(
       sub.add_option("--up", a->up, "Up axis of the file: auto, y or z")->check(CLI::IsMember({"auto", "y", "z"}));
       sub.add_option("--scale", a->scale, "File units to metres")->check(CLI::PositiveNumber);
       sub.add_flag("--no-goals", a->no_goals, "Skip the goal proposals");
+      sub.add_flag("--no-poses", a->no_poses, "Skip the full-body goal poses (no dataset needed)");
       return [a] { return Run(*a); };
     });
 
