@@ -8,14 +8,7 @@ using namespace dip;
 
 namespace {
 
-at::Tensor RestJointsTensor() {
-  auto t = torch::zeros({kNumJoints, 3}, torch::kDouble);
-  for (int j = 0; j < kNumJoints; ++j) {
-    auto p = RestPosition(j);
-    for (int a = 0; a < 3; ++a) t[j][a] = p[a];
-  }
-  return t;
-}
+at::Tensor RestJointsTensor() { return SkeletonRestJoints(torch::kDouble); }
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 // ASF/AMC reader: CMU and HDM05 skeletons, units, the Acclaim rotation convention,
 // quirks (CRLF, Latin-1, unwrapped angles, missing bones) and error messages.
+#include "tests/error_of.h"
 #include "tests/temp_files.h"
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -59,14 +60,7 @@ double Dist(const Vec3& a, const Vec3& b) {
 // The first AMC frame of `path` with only a root line: every bone at zero (rest pose).
 std::string RestAmc() { return "#!OML:ASF x\n:FULLY-SPECIFIED\n:DEGREES\n1\nroot 0 0 0 0 0 0\n"; }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
+using dip_test::ErrorOf;
 
 }  // namespace
 

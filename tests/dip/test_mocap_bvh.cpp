@@ -1,5 +1,6 @@
 // BVH reader and writer: channel orders, End Sites, units, cgspeed quirks, the round trip
 // write -> read, and error messages.
+#include "tests/error_of.h"
 #include "tests/temp_files.h"
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -52,14 +53,7 @@ double MaxDiff(const Mat3& a, const Mat3& b) {
   return d;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
+using dip_test::ErrorOf;
 
 // Largest position and rotation difference between two motions, joints matched by name.
 std::pair<double, double> Compare(const MocapMotion& a, const MocapMotion& b) {

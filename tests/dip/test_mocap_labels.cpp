@@ -1,4 +1,5 @@
 // Label table reader: columns by header name, types, paths, and error messages.
+#include "tests/error_of.h"
 #include "tests/temp_files.h"
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -29,14 +30,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   return Remember(path.string());
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
+using dip_test::ErrorOf;
 
 }  // namespace
 

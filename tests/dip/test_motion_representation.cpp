@@ -15,12 +15,7 @@ using namespace dip;
 
 namespace {
 
-at::Tensor Rest() {
-  auto t = torch::zeros({kNumJoints, 3}, torch::kDouble);
-  for (int j = 0; j < kNumJoints; ++j)
-    for (int a = 0; a < 3; ++a) t[j][a] = RestPosition(j)[a];
-  return t;
-}
+at::Tensor Rest() { return SkeletonRestJoints(torch::kDouble); }
 
 // A standing body facing +y at the origin, with a random pose on top.
 at::Tensor RandomMotion(int frames, int seed) {
